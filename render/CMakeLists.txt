@@ -15,6 +15,7 @@ add_library(opnavsim_render
   detector_stages.cpp
   exposure.cpp
   hapke_model.cpp
+  hapke_kernel.cpp
   fits_file.cpp
   image_writers.cpp
   psf.cpp

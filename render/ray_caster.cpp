@@ -16,6 +16,7 @@
 #include "opnavsim/constants.hpp"
 #include "opnavsim/error.hpp"
 #include "opnavsim/random_stream.hpp"
+#include "render/reflectance_models.hpp"
 
 namespace opnavsim::render {
 
@@ -301,9 +302,11 @@ RayContext make_context(const Eigen::Vector3d& org, const Eigen::Vector3d& dir, 
 struct BodyShading {
   const LambertReflectance* lambert = nullptr;
   const LommelSeeligerReflectance* lommel_seeliger = nullptr;
+  const HapkeReflectance* hapke = nullptr;
   explicit BodyShading(const ReflectanceModel& model)
       : lambert(dynamic_cast<const LambertReflectance*>(&model)),
-        lommel_seeliger(dynamic_cast<const LommelSeeligerReflectance*>(&model)) {}
+        lommel_seeliger(dynamic_cast<const LommelSeeligerReflectance*>(&model)),
+        hapke(dynamic_cast<const HapkeReflectance*>(&model)) {}
 };
 
 void check_pose(const std::string& who, const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
@@ -773,6 +776,8 @@ struct RayCaster::Impl {
       r = how.lommel_seeliger->lit_value(cos_i, cos_e, albedo_scale);
     } else if (how.lambert != nullptr) {
       r = how.lambert->lit_value(cos_i, albedo_scale);
+    } else if (how.hapke != nullptr) {
+      r = how.hapke->lit_value(cos_i, cos_e, std::clamp(-s.dot(dir), -1.0, 1.0), albedo_scale);
     } else {
       PhotometricGeometry g;  // all three vectors are already unit
       g.normal = hit.normal;

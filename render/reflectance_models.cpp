@@ -187,7 +187,7 @@ std::unique_ptr<ReflectanceModel> ExponentialLommelSeeligerReflectance::with_par
 // --- Hapke ------------------------------------------------------------------------------------
 
 HapkeReflectance::HapkeReflectance(std::string version, HapkeParameters parameters)
-    : version_(std::move(version)), parameters_(parameters) {
+    : version_(std::move(version)), parameters_(parameters), kernel_(parameters) {
   parameters_.validate();
 }
 
@@ -195,11 +195,9 @@ double HapkeReflectance::reflectance(const PhotometricGeometry& geometry, double
                                      ReflectanceDerivatives* d) const {
   reset(d, HapkeParameters::parameter_names().size());
   if (geometry.cos_i <= 0.0 || geometry.cos_e <= 0.0) return 0.0;
+  if (d == nullptr) return lit_value(geometry.cos_i, geometry.cos_e, geometry.cos_g, albedo_scale);
   HapkeParameters p = parameters_;
-  // The map scales w; w must stay below 1 (the H-functions need √(1 − w)).
-  constexpr double kMaxW = 0.999999;
-  p.w = std::min(p.w * albedo_scale, kMaxW);
-  if (d == nullptr) return hapke_reflectance(p, geometry.i, geometry.e, geometry.g);
+  p.w = scaled_w(albedo_scale);
   const HapkeDerivatives h = hapke_reflectance_derivatives(p, geometry.i, geometry.e, geometry.g);
   d->dr_di = h.dr_di, d->dr_de = h.dr_de, d->dr_dg = h.dr_dg;
   d->dr_dparameters = h.dr_dparameters;

@@ -4,12 +4,14 @@
 // factory that builds any model from its name and named parameters, which the scenario loader
 // feeds from YAML (`reflectance: {model: hapke2012, w: ..., ...}`).
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "render/hapke_kernel.hpp"
 #include "render/hapke_model.hpp"
 #include "render/reflectance.hpp"
 
@@ -91,10 +93,22 @@ class HapkeReflectance final : public ReflectanceModel {
   std::unique_ptr<ReflectanceModel> with_parameters(
       const std::vector<double>& values) const override;
   const HapkeParameters& hapke_parameters() const { return parameters_; }
+  // r on the lit, visible side (μ0 > 0, μ > 0) from the three cosines alone, what reflectance()
+  // returns there; non-virtual for the renderer's per-sample loop (no angles, no allocation).
+  double lit_value(double mu0, double mu, double cos_g, double albedo_scale) const {
+    return kernel_(scaled_w(albedo_scale), mu0, mu, cos_g);
+  }
 
  private:
+  // The map scales w; w must stay below 1 (the H-functions need √(1 − w)).
+  static constexpr double kMaxW = 0.999999;
+  double scaled_w(double albedo_scale) const {
+    return std::min(parameters_.w * albedo_scale, kMaxW);
+  }
+
   std::string version_;
   HapkeParameters parameters_;
+  HapkeKernel kernel_;
 };
 
 // A model by name with named parameters, as a scenario gives it. Angles are in degrees in keys

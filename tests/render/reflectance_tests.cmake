@@ -3,6 +3,7 @@ find_package(TIFF REQUIRED)
 opnavsim_test(test_reflectance
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/test_h_function.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_hapke_kernel.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_hapke_model.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_photometric_laws.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_reflectance_models.cpp
