@@ -287,9 +287,11 @@ PositionMeasurement horizonFromEllipse(const Camera& cam, const Ellipse& ellipse
       j.col(k) = (solveEllipse(cam, ep, A, o).r - solveEllipse(cam, em, A, o).r) / (2.0 * step);
     }
     out.P_cam = j * (*cov) * j.transpose();
-    const ShapeTest shape = shapeConsistency(cam, ellipse, A, o, *cov);
-    out.shape_chi2 = shape.chi2;
-    out.shape_dof = shape.dof;
+    if (o.shape_test) {
+      const ShapeTest shape = shapeConsistency(cam, ellipse, A, o, *cov);
+      out.shape_chi2 = shape.chi2;
+      out.shape_dof = shape.dof;
+    }
   }
   return out;
 }

@@ -94,6 +94,9 @@ struct EllipseOpnavOptions {
   // (Christian §4.7.2: the spread of Eq 4.85 flags the partial-limb failure of Fig 4.24);
   // >= 1 disables the test.
   double shape_gate_probability = 0.999;
+  // Compute shape_chi2 (given a covariance): 11 Eq 4.85 solves and a limb_samples² eigen-
+  // decomposition, so callers that do not gate on it switch it off.
+  bool shape_test = true;
   void validate() const;
 };
 

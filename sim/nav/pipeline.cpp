@@ -280,11 +280,15 @@ NavigationResult runNavigation(const NavigationFrame& f, const PipelineOptions& 
     res.fit = o.fit;
     res.opnav = o.opnav;
     try {
+      // The limb the prior predicts (pinhole pixels): the circle test, the ESF-LS axis ratio and
+      // the arc fraction are all taken against it.
+      const Eigen::Matrix3d body_shape_cam =
+          f.R_cam_body * f.body.shapeMatrix() * f.R_cam_body.transpose();
+      const std::optional<Ellipse> prior_limb =
+          conicToEllipse(predictedLimbConic(cam, f.prior_r_cam, body_shape_cam));
       {
         // A limb far from a circle (oblate body, off axis) defeats a circle fit.
-        const Eigen::Matrix3d A = f.R_cam_body * f.body.shapeMatrix() * f.R_cam_body.transpose();
-        if (const auto pred = conicToEllipse(predictedLimbConic(cam, f.prior_r_cam, A)))
-          res.predicted_circle_deviation_px = pred->a - pred->b;
+        if (prior_limb) res.predicted_circle_deviation_px = prior_limb->a - prior_limb->b;
         const bool circle_fit = o.fit == LimbFit::kCircle || o.fit == LimbFit::kCircleSigmoid;
         if (circle_fit && o.max_circle_deviation_px > 0.0 &&
             res.predicted_circle_deviation_px > o.max_circle_deviation_px) {
@@ -374,11 +378,8 @@ NavigationResult runNavigation(const NavigationFrame& f, const PipelineOptions& 
             res.limb_ellipse = s.ellipse;
             cov = circleParameterCovariance(Eigen::Matrix3d(s.covariance));
           } else {
-            // Axis ratio from the limb the prior predicts (pinhole pixels).
-            const Eigen::Matrix3d A =
-                f.R_cam_body * f.body.shapeMatrix() * f.R_cam_body.transpose();
-            const auto pred = conicToEllipse(predictedLimbConic(cam, f.prior_r_cam, A));
-            const double rho = pred ? pred->b / pred->a : 1.0;
+            // Axis ratio from the limb the prior predicts.
+            const double rho = prior_limb ? prior_limb->b / prior_limb->a : 1.0;
             s = fitEllipseSigmoid(img, init, rho, und, so);
             if (!s.converged) throw InputError("ESF-LS did not converge");
             res.limb_ellipse = s.ellipse;
@@ -395,13 +396,9 @@ NavigationResult runNavigation(const NavigationFrame& f, const PipelineOptions& 
         }
       }
       res.limb_points = used;
-      {
-        // Around the limb the prior predicts: an ellipse fitted to a short arc can be any size.
-        const Eigen::Matrix3d A = f.R_cam_body * f.body.shapeMatrix() * f.R_cam_body.transpose();
-        const auto predicted = conicToEllipse(predictedLimbConic(cam, f.prior_r_cam, A));
-        res.limb_fraction = ellipseArcFraction(predicted ? *predicted : *res.limb_ellipse,
-                                               undistortPixels(cam, used));
-      }
+      // Around the limb the prior predicts: an ellipse fitted to a short arc can be any size.
+      res.limb_fraction = ellipseArcFraction(prior_limb ? *prior_limb : *res.limb_ellipse,
+                                             undistortPixels(cam, used));
       // A five-parameter ellipse whose centre and axes the limb points alone determine.
       const bool free_ellipse =
           res.fit == LimbFit::kEllipse ||
@@ -423,9 +420,10 @@ NavigationResult runNavigation(const NavigationFrame& f, const PipelineOptions& 
         } else if (res.opnav == OpnavMethod::kChristianRobinson) {
           res.position = christianRobinson(cam, used, f.R_cam_body, f.body, o.christian_robinson);
         } else {
-          res.position = horizonFromEllipse(cam, *res.limb_ellipse, f.R_cam_body, f.body, cov,
-                                            o.ellipse_opnav);
           const double gate = o.ellipse_opnav.shape_gate_probability;
+          EllipseOpnavOptions eo = o.ellipse_opnav;
+          eo.shape_test = free_ellipse && gate < 1.0;  // a circle is an image by construction
+          res.position = horizonFromEllipse(cam, *res.limb_ellipse, f.R_cam_body, f.body, cov, eo);
           const auto& m = *res.position;
           if (free_ellipse && gate < 1.0 && m.shape_dof > 0 &&
               m.shape_chi2 > chiSquaredQuantile(m.shape_dof, gate))
