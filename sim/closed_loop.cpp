@@ -270,6 +270,7 @@ class ClosedLoop {
       if (u.accepted) {
         ++summary_.measurements_accepted;
         nis_sum_ += u.nis;
+        summary_.nis_dimension += static_cast<std::size_t>(u.innovation.size());
       } else {
         ++summary_.measurements_rejected;
       }
@@ -310,8 +311,14 @@ class ClosedLoop {
       out.anees_lower = interval.lower;
       out.anees_upper = interval.upper;
     }
-    if (out.measurements_accepted > 0)
+    if (out.measurements_accepted > 0) {
       out.mean_nis = nis_sum_ / static_cast<double>(out.measurements_accepted);
+      const nav::Chi2Interval interval =
+          nav::chiSquaredInterval(static_cast<double>(out.nis_dimension), 0.95,
+                                  static_cast<int>(out.measurements_accepted));
+      out.nis_lower = interval.lower;
+      out.nis_upper = interval.upper;
+    }
     return out;
   }
 
@@ -383,6 +390,13 @@ json summary_json(const Scenario& s, const ClosedLoopOptions& o, const ClosedLoo
             {"interval_95", {r.anees_lower, r.anees_upper}},
             {"consistent", r.anees >= r.anees_lower && r.anees <= r.anees_upper}}},
           {"mean_nis", r.mean_nis},
+          {"nis",
+           {{"mean", r.mean_nis},
+            {"updates", r.measurements_accepted},
+            {"dimension", r.nis_dimension},
+            {"interval_95", {r.nis_lower, r.nis_upper}},
+            {"consistent", r.measurements_accepted > 0 && r.mean_nis >= r.nis_lower &&
+                               r.mean_nis <= r.nis_upper}}},
           {"seconds", r.seconds}};
 }
 
@@ -440,7 +454,7 @@ ClosedLoopSummary run_closed_loop(const Scenario& scenario, const ClosedLoopOpti
 }
 
 std::string format_summary(const ClosedLoopSummary& r) {
-  char buffer[1024];
+  char buffer[2048];
   std::string reasons;
   for (const auto& [reason, count] : r.not_measured)
     reasons += "\n  not measured: " + std::to_string(count) + " × " + reason;
@@ -448,13 +462,15 @@ std::string format_summary(const ClosedLoopSummary& r) {
                 "frames processed: %zu; measurements accepted %zu, rejected by the gate %zu%s\n"
                 "position error: RMS %.3f km, final %.3f km (1-sigma %.3f km)\n"
                 "velocity error: RMS %.4f m/s, final %.4f m/s\n"
-                "ANEES (r, v): %.2f, 95%% interval [%.2f, %.2f]; mean NIS %.2f\n"
+                "ANEES (r, v): %.2f, 95%% interval [%.2f, %.2f] (frames of one run are correlated: "
+                "indicative)\n"
+                "mean NIS: %.2f over %zu updates, 95%% interval [%.2f, %.2f]\n"
                 "time: %.1f s\n",
                 r.frames, r.measurements_accepted, r.measurements_rejected, reasons.c_str(),
                 r.rms_position_error_m / 1e3, r.final_position_error_m / 1e3,
                 r.final_position_sigma_m / 1e3, r.rms_velocity_error_m_s,
                 r.final_velocity_error_m_s, r.anees, r.anees_lower, r.anees_upper, r.mean_nis,
-                r.seconds);
+                r.measurements_accepted, r.nis_lower, r.nis_upper, r.seconds);
   return buffer;
 }
 

@@ -52,6 +52,12 @@ struct ClosedLoopSummary {
   double anees = 0.0;                           // mean NEES of (r, v) over the frames
   double anees_lower = 0.0, anees_upper = 0.0;  // 95% χ² interval of that mean
   double mean_nis = 0.0;                        // over the accepted updates
+  // The innovations of a consistent filter are white, so the sum of one run's NIS is
+  // χ²(Σ update dimensions): unlike the ANEES interval (one trajectory's errors are correlated
+  // from frame to frame), this interval is exact in a single run (Bar-Shalom, Li & Kirubarajan
+  // 2001, §5.4.2, the time-average NIS test).
+  std::size_t nis_dimension = 0;            // Σ of the accepted updates' dimensions
+  double nis_lower = 0.0, nis_upper = 0.0;  // 95% χ² interval of mean_nis
   double seconds = 0.0;
 };
 

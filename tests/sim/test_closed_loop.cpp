@@ -175,6 +175,18 @@ TEST_F(ClosedLoop, SummaryJsonAgreesWithTheRun) {
   EXPECT_DOUBLE_EQ(j.at("final_position_error_m").get<double>(),
                    summary_[0].final_position_error_m);
   EXPECT_DOUBLE_EQ(j["nees"]["anees"].get<double>(), summary_[0].anees);
+  // Every update here is a 3-D position fix, so the time-average NIS interval is that of
+  // χ²(3 n)/n.
+  const auto n = j["nis"]["updates"].get<std::size_t>();
+  ASSERT_EQ(n, summary_[0].measurements_accepted);
+  ASSERT_GT(n, 0u);
+  EXPECT_EQ(j["nis"]["dimension"].get<std::size_t>(), 3 * n);
+  const double dn = static_cast<double>(n);
+  EXPECT_NEAR(j["nis"]["interval_95"][0].get<double>(),
+              nav::chiSquaredQuantile(3.0 * dn, 0.025) / dn, 1e-12);
+  EXPECT_NEAR(j["nis"]["interval_95"][1].get<double>(),
+              nav::chiSquaredQuantile(3.0 * dn, 0.975) / dn, 1e-12);
+  EXPECT_DOUBLE_EQ(j["nis"]["mean"].get<double>(), summary_[0].mean_nis);
 }
 
 TEST_F(ClosedLoop, SameBitsWhateverTheJobs) {
