@@ -1,6 +1,7 @@
 // Reflectance evaluations per second for each model, and the cost of Hapke with roughness in a
 // full render (1024², 16 samples per pixel, shadow rays) against Lommel–Seeliger, in one run.
-// Goal (issue 5): the Hapke render takes at most 2× the Lommel–Seeliger one.
+// Goal (issue 5): the Hapke render takes at most 2× the Lommel–Seeliger one. And the cosine-form
+// Hapke kernel against the angle-form reference it replaced in the render loop.
 //
 //   bench_reflectance --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -79,6 +80,23 @@ void evaluations(benchmark::State& state) {
       static_cast<double>(state.iterations() * gs.size()), benchmark::Counter::kIsRate);
 }
 
+// The angle-form reference hapke_reflectance() (what reflectance() called before the render
+// loop's cosine-form HapkeKernel), on the same geometries as evaluations/7: the kernel's speed-up
+// is the ratio of the two in one run.
+void hapke2012_reference_form(benchmark::State& state) {
+  const auto m = std::dynamic_pointer_cast<const HapkeReflectance>(model(7));
+  const HapkeParameters& p = m->hapke_parameters();
+  const auto gs = geometries();
+  double sink = 0.0;
+  for (auto _ : state) {
+    for (const auto& g : gs)
+      sink += hapke_reflectance(p, g.i, g.e, g.g);
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["evals/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * gs.size()), benchmark::Counter::kIsRate);
+}
+
 // The Moon filling most of a 1024² frame at 60° phase.
 void render_moon(benchmark::State& state) {
   Scene scene;
@@ -107,6 +125,7 @@ void render_moon(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(evaluations)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}});
+BENCHMARK(hapke2012_reference_form);
 BENCHMARK(render_moon)->Arg(1)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 BENCHMARK_MAIN();
