@@ -271,6 +271,8 @@ class ClosedLoop {
         ++summary_.measurements_accepted;
         nis_sum_ += u.nis;
         summary_.nis_dimension += static_cast<std::size_t>(u.innovation.size());
+        summary_.update_scores.push_back(
+            {f.info.index, u.nis, static_cast<int>(u.innovation.size())});
       } else {
         ++summary_.measurements_rejected;
       }
@@ -287,7 +289,9 @@ class ClosedLoop {
     // The frame's score, after all its updates.
     const Eigen::Matrix<double, 6, 1> e = filter_->state().head<6>() - truth6(f);
     const Eigen::MatrixXd P = filter_->covariance().topLeftCorner<6, 6>();
-    nees_sum_ += nav::normalizedSquaredError(e, P);
+    const double nees = nav::normalizedSquaredError(e, P);
+    nees_sum_ += nees;
+    summary_.frame_scores.push_back({f.info.index, t, nees});
     position_sq_ += e.head<3>().squaredNorm();
     velocity_sq_ += e.tail<3>().squaredNorm();
     ++summary_.frames;

@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/image_set.hpp"
 #include "sim/scenario.hpp"
@@ -37,6 +38,18 @@ struct ClosedLoopOptions {
   int jobs = 0;             // frames rendered at once; 0: TBB's default concurrency
   std::uint64_t run = 0;    // Monte Carlo run (0: nominal); seeds the dispersions and the errors
   std::FILE* log = stderr;  // one line per frame; none when null
+};
+
+// One frame's score and one accepted update's, for Monte Carlo aggregation (monte_carlo.hpp).
+struct FrameScore {
+  std::size_t frame = 0;
+  double epoch_tdb_s = 0.0;
+  double nees = 0.0;  // (r, v), after the frame's updates
+};
+struct UpdateScore {
+  std::size_t frame = 0;
+  double nis = 0.0;
+  int dimension = 0;
 };
 
 struct ClosedLoopSummary {
@@ -59,6 +72,8 @@ struct ClosedLoopSummary {
   std::size_t nis_dimension = 0;            // Σ of the accepted updates' dimensions
   double nis_lower = 0.0, nis_upper = 0.0;  // 95% χ² interval of mean_nis
   double seconds = 0.0;
+  std::vector<FrameScore> frame_scores;    // in frame order (a few bytes a frame)
+  std::vector<UpdateScore> update_scores;  // the accepted updates, in order
 };
 
 // Throws InputError (before anything is written) for a bad range, a scenario without a

@@ -18,6 +18,7 @@
 #include "sim/nav/consistency.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scenario_parsing.hpp"
+#include "support/csv_rows.hpp"
 #include "support/data_files.hpp"
 
 namespace opnavsim::sim {
@@ -27,35 +28,10 @@ namespace fs = std::filesystem;
 const fs::path kSource = OPNAVSIM_SOURCE_DIR;
 const fs::path kScenario = kSource / "tests/sim/fixtures/closed_loop_moon.yaml";
 
+using test::CsvRow;
+using test::read_csv;
 std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-struct CsvRow {
-  std::map<std::string, std::string> field;
-  double number(const std::string& key) const { return std::stod(field.at(key)); }
-};
-
-std::vector<CsvRow> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  for (std::stringstream h(line); std::getline(h, line, ',');)
-    header.push_back(line);
-  std::vector<CsvRow> rows;
-  for (std::string text; std::getline(in, text);) {
-    CsvRow row;
-    std::stringstream s(text);
-    for (const auto& key : header) {
-      std::string value;
-      std::getline(s, value, ',');
-      row.field[key] = value;
-    }
-    rows.push_back(row);
-  }
-  return rows;
+  return test::file_bytes(p);
 }
 
 class ClosedLoop : public ::testing::Test {
