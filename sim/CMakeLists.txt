@@ -16,6 +16,7 @@ add_library(opnavsim_sim
   spacecraft_dynamics.cpp
   atomic_file.cpp
   closed_loop.cpp
+  monte_carlo.cpp
   limb_reflectance.cpp
 )
 add_library(opnavsim::sim ALIAS opnavsim_sim)

@@ -7,6 +7,7 @@ add_executable(opnavsim
   generate_ephemeris_command.cpp
   render_command.cpp
   run_command.cpp
+  monte_carlo_command.cpp
   nav_command.cpp
   nav_image_reader.cpp
   initial_conditions_file.cpp

@@ -15,6 +15,7 @@ Action add_propagate_command(CLI::App& app);
 Action add_generate_ephemeris_command(CLI::App& app);
 Action add_render_command(CLI::App& app);
 Action add_run_command(CLI::App& app);
+Action add_monte_carlo_command(CLI::App& app);
 Action add_nav_command(CLI::App& app);
 
 }  // namespace opnavsim::tools

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(opnavsim::tools::add_generate_ephemeris_command(app));
   add(opnavsim::tools::add_render_command(app));
   add(opnavsim::tools::add_run_command(app));
+  add(opnavsim::tools::add_monte_carlo_command(app));
   add(opnavsim::tools::add_nav_command(app));
 
   try {

@@ -7,7 +7,7 @@ add_dependencies(test_sim opnavsim)
 
 # Image sets: rendering a few frames of the shipped scenarios (seconds each, release build).
 opnavsim_test(test_sim_render
-  SOURCES test_image_set.cpp test_scenarios_render.cpp test_closed_loop.cpp
+  SOURCES test_image_set.cpp test_scenarios_render.cpp test_closed_loop.cpp test_monte_carlo.cpp
     test_motion_blur.cpp
   LIBS opnavsim::sim PkgConfig::CFITSIO nlohmann_json::nlohmann_json)
 target_include_directories(test_sim_render PRIVATE ${CMAKE_SOURCE_DIR}/tests)
