@@ -291,7 +291,8 @@ class ClosedLoop {
     const Eigen::MatrixXd P = filter_->covariance().topLeftCorner<6, 6>();
     const double nees = nav::normalizedSquaredError(e, P);
     nees_sum_ += nees;
-    summary_.frame_scores.push_back({f.info.index, t, nees});
+    summary_.frame_scores.push_back(
+        {f.info.index, t, nees, e.head<3>().norm(), std::sqrt(P.topLeftCorner<3, 3>().trace())});
     position_sq_ += e.head<3>().squaredNorm();
     velocity_sq_ += e.tail<3>().squaredNorm();
     ++summary_.frames;

@@ -45,6 +45,8 @@ struct FrameScore {
   std::size_t frame = 0;
   double epoch_tdb_s = 0.0;
   double nees = 0.0;  // (r, v), after the frame's updates
+  double position_error_m = 0.0;
+  double position_sigma_m = 0.0;  // sqrt(trace P_rr)
 };
 struct UpdateScore {
   std::size_t frame = 0;

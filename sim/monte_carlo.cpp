@@ -25,11 +25,13 @@ std::string run_directory_name(std::uint64_t run) {
 std::string consistency_csv(const MonteCarloSummary& s) {
   std::ostringstream out;
   out.precision(15);
-  out << "frame,epoch_tdb_s,runs,anees,anees_lower,anees_upper,anees_inside,nis_runs,anis,"
-         "anis_dimension,anis_lower,anis_upper,anis_inside\n";
+  out << "frame,epoch_tdb_s,runs,rms_position_error_km,rms_position_sigma_km,anees,anees_lower,"
+         "anees_upper,anees_inside,nis_runs,anis,anis_dimension,anis_lower,anis_upper,"
+         "anis_inside\n";
   for (const MonteCarloFrame& f : s.frames) {
-    out << f.frame << ',' << f.epoch_tdb_s << ',' << f.nees.runs << ',' << f.nees.average << ','
-        << f.nees.bounds.lower << ',' << f.nees.bounds.upper << ','
+    out << f.frame << ',' << f.epoch_tdb_s << ',' << f.nees.runs << ','
+        << f.rms_position_error_m / 1e3 << ',' << f.rms_position_sigma_m / 1e3 << ','
+        << f.nees.average << ',' << f.nees.bounds.lower << ',' << f.nees.bounds.upper << ','
         << (f.nees.bounds.contains(f.nees.average) ? 1 : 0) << ',' << f.nis.runs << ',';
     if (f.nis.runs > 0) {
       out << f.nis.average << ',' << f.nis.dimension << ',' << f.nis.bounds.lower << ','
@@ -93,7 +95,8 @@ MonteCarloSummary run_monte_carlo(const Scenario& scenario, const MonteCarloOpti
   MonteCarloSummary out;
   out.runs = runs;
   out.confidence = o.confidence;
-  std::vector<FrameScore> first_frames;  // the frame list, from run first_run
+  std::vector<FrameScore> first_frames;    // the frame list, from run first_run
+  std::vector<double> error_sq, sigma_sq;  // per frame, summed over the runs
   std::optional<nav::ConsistencyAccumulator> nees, nis;
   double position_sq_sum = 0.0, final_sq_sum = 0.0;
   std::size_t position_frames = 0;
@@ -110,6 +113,8 @@ MonteCarloSummary run_monte_carlo(const Scenario& scenario, const MonteCarloOpti
       first_frames = r.frame_scores;
       nees.emplace(static_cast<int>(first_frames.size()));
       nis.emplace(static_cast<int>(first_frames.size()));
+      error_sq.assign(first_frames.size(), 0.0);
+      sigma_sq.assign(first_frames.size(), 0.0);
     }
     // Every run has the scenario's schedule, so its frames line up with the first run's.
     if (r.frame_scores.size() != first_frames.size())
@@ -117,8 +122,11 @@ MonteCarloSummary run_monte_carlo(const Scenario& scenario, const MonteCarloOpti
                        std::to_string(r.frame_scores.size()) + " frames, run " +
                        std::to_string(o.first_run) + " " + std::to_string(first_frames.size()));
     const std::size_t begin = first_frames.empty() ? 0 : first_frames.front().frame;
-    for (const FrameScore& f : r.frame_scores)
+    for (const FrameScore& f : r.frame_scores) {
       nees->add(static_cast<int>(f.frame - begin), f.nees, 6);
+      error_sq[f.frame - begin] += f.position_error_m * f.position_error_m;
+      sigma_sq[f.frame - begin] += f.position_sigma_m * f.position_sigma_m;
+    }
     for (const UpdateScore& u : r.update_scores)
       nis->add(static_cast<int>(u.frame - begin), u.nis, u.dimension);
     position_sq_sum += r.rms_position_error_m * r.rms_position_error_m *
@@ -142,8 +150,9 @@ MonteCarloSummary run_monte_carlo(const Scenario& scenario, const MonteCarloOpti
   const auto nees_epochs = nees->perEpoch(o.confidence);
   const auto nis_epochs = nis->perEpoch(o.confidence);
   for (std::size_t i = 0; i < first_frames.size(); ++i)
-    out.frames.push_back(
-        {first_frames[i].frame, first_frames[i].epoch_tdb_s, nees_epochs[i], nis_epochs[i]});
+    out.frames.push_back({first_frames[i].frame, first_frames[i].epoch_tdb_s, nees_epochs[i],
+                          nis_epochs[i], std::sqrt(error_sq[i] / runs),
+                          std::sqrt(sigma_sq[i] / runs)});
   out.nees_fraction_inside = nees->fractionInside(o.confidence);
   out.nis_fraction_inside = nis->fractionInside(o.confidence);
   out.nis_overall = nis->overall(o.confidence);

@@ -41,8 +41,11 @@ struct MonteCarloFrame {
   std::size_t frame = 0;
   double epoch_tdb_s = 0.0;
   nav::ConsistencyAccumulator::EpochStatistic nees;  // over the runs, (r, v)
-  nav::ConsistencyAccumulator::EpochStatistic
-      nis;  // over the runs' accepted updates (runs 0: none)
+  nav::ConsistencyAccumulator::EpochStatistic nis;   // the runs' accepted updates (may be none)
+  // The classic Monte Carlo plot: the position error's RMS over the runs against the filter's
+  // own RMS 1σ, sqrt(mean trace P_rr); they agree for a true covariance.
+  double rms_position_error_m = 0.0;
+  double rms_position_sigma_m = 0.0;
 };
 
 struct MonteCarloSummary {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "opnavsim/error.hpp"
@@ -72,10 +73,17 @@ TEST_F(ClosedLoopMonteCarlo, AveragesTheRunsFrameByFrame) {
   }
   const nav::Chi2Interval nees_interval = nav::chiSquaredInterval(6.0 * kRuns, 0.95, kRuns);
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    double nees = 0.0, nis = 0.0;
+    double nees = 0.0, nis = 0.0, error_sq = 0.0, sigma_sq = 0.0;
     int updates = 0;
     for (const auto& run : runs) {
       nees += run[k].number("nees");
+      for (const char* axis : {"x", "y", "z"}) {
+        const double d = run[k].number(std::string("est_") + axis + "_km") -
+                         run[k].number(std::string("truth_") + axis + "_km");
+        const double sigma = run[k].number(std::string("sigma_") + axis + "_km");
+        error_sq += d * d;
+        sigma_sq += sigma * sigma;
+      }
       if (run[k].field.at("status") == "accepted") {
         nis += run[k].number("nis");
         ++updates;
@@ -84,6 +92,9 @@ TEST_F(ClosedLoopMonteCarlo, AveragesTheRunsFrameByFrame) {
     const test::CsvRow& row = rows[k];
     EXPECT_EQ(row.number("runs"), kRuns);
     EXPECT_NEAR(row.number("anees"), nees / kRuns, 1e-12 * nees / kRuns) << "frame " << k;
+    // estimates.csv carries 15 figures of km-sized numbers: the difference keeps ~1e-9 km.
+    EXPECT_NEAR(row.number("rms_position_error_km"), std::sqrt(error_sq / kRuns), 1e-8);
+    EXPECT_NEAR(row.number("rms_position_sigma_km"), std::sqrt(sigma_sq / kRuns), 1e-9);
     EXPECT_NEAR(row.number("anees_lower"), nees_interval.lower, 1e-12);
     EXPECT_NEAR(row.number("anees_upper"), nees_interval.upper, 1e-12);
     ASSERT_EQ(row.number("nis_runs"), updates) << "frame " << k;
