@@ -151,31 +151,32 @@ Ellipse refineEllipseGeometric(const Ellipse& initial, std::span<const Eigen::Ve
   const auto n = static_cast<Eigen::Index>(pts.size());
   if (n < 6) return initial;
   Eigen::Matrix<double, 5, 1> q = regularEllipseParameters(initial);
-  Eigen::VectorXd d(n);
   const auto ellipse_of = [](const Eigen::VectorXd& x) {
     return ellipseFromRegularParameters(Eigen::Matrix<double, 5, 1>(x));
   };
-  for (int it = 0; it < max_iterations; ++it) {
-    const Ellipse e = ellipseFromRegularParameters(q);
+  const auto distances = [&](const Ellipse& e) {
+    Eigen::VectorXd out(n);
     for (Eigen::Index i = 0; i < n; ++i)
-      d(i) = ellipseSignedDistance(e, pts[static_cast<std::size_t>(i)]);
+      out(i) = ellipseSignedDistance(e, pts[static_cast<std::size_t>(i)]);
+    return out;
+  };
+  Eigen::VectorXd d = distances(ellipseFromRegularParameters(q));
+  for (int it = 0; it < max_iterations; ++it) {
+    const double a = ellipseFromRegularParameters(q).a;
     const Eigen::MatrixXd j = orthogonalDistanceJacobian(
-        ellipse_of, q, Eigen::VectorXd::Constant(5, 1e-5 * std::max(1.0, e.a)), pts);
+        ellipse_of, q, Eigen::VectorXd::Constant(5, 1e-5 * std::max(1.0, a)), pts);
     Eigen::Matrix<double, 5, 1> step = j.colPivHouseholderQr().solve(-d);
     if (!step.allFinite()) break;
-    // Backtracking: a Gauss-Newton step on a short arc can overshoot.
+    // Backtracking: a Gauss-Newton step on a short arc can overshoot. The accepted step's
+    // distances are the next iteration's residuals.
     bool better = false;
     for (int halving = 0; halving < 8; ++halving) {
       const Eigen::Matrix<double, 5, 1> next = q + step;
       if (next(2) - std::hypot(next(3), next(4)) > 0.0) {
-        const Ellipse en = ellipseFromRegularParameters(next);
-        double cost = 0.0;
-        for (const auto& x : pts) {
-          const double di = ellipseSignedDistance(en, x);
-          cost += di * di;
-        }
-        if (cost <= d.squaredNorm()) {
+        Eigen::VectorXd dn = distances(ellipseFromRegularParameters(next));
+        if (dn.squaredNorm() <= d.squaredNorm()) {
           q = next;
+          d = std::move(dn);
           better = true;
           break;
         }
